@@ -177,3 +177,35 @@ def test_measured_topography_of_one_tooth(spur):
     assert alone3.sum() > 0 and len({int(m) // 21 for m in np.nonzero(alone3)[0]}) == 7
     assert np.max(np.abs(nlte[alone3] - 2e-6)) < 1e-18
     assert np.max(np.abs(nlte[~alone3])) < 1e-18
+
+
+def test_error_gaps_equal_the_tooth_deviations_point_by_point(pair, setup):
+    """The gaps of :func:`error_gaps` (per-tooth coefficients times shape functions, one matrix product per grid
+    pair) equal the deviations evaluated point by point with ``ToothDeviations.flank`` and ``pitch_offset``
+    and the runouts, for grade-5 errors on both gears, a runout and a measured (non-uniform) topography."""
+    from geardyn.gear import Topography, ToothTopography
+    from geardyn.mesh import error_gaps
+    from geardyn.mesh.error_gaps import tooth_pairs
+
+    w = pair.wheel
+    rr = np.array([w.start_active_roll - 1e-3, w.end_active_roll + 1e-3])
+    topo = Topography(rr, np.array([-0.03, 0.03]), np.array([[0.0, 1e-6], [3e-6, -2e-6]]))
+    devs = {"pinion": realise(GearErrors(accuracy_grade=5, seed=3, runout=4e-6, runout_phase=0.3), pair.pinion, 0),
+            "wheel": realise(GearErrors(accuracy_grade=5, seed=4, topography=(ToothTopography(5, topo),)), w, 1)}
+    meshes = np.array([0, 3, 5, 6, 40, 146])
+    g = error_gaps(pair, setup.grid, setup.zone, devs, 2e-5, meshes)
+    grid, s1 = setup.grid, setup.zone.roll
+    tp, tw = tooth_pairs(pair, meshes, grid.n_pairs)
+    rb1, rb2 = pair.pinion.base_radius, pair.wheel.base_radius
+    ref = np.zeros_like(g)
+    for a, m in enumerate(meshes):
+        th1 = (m * grid.base_pitch + grid.mesh_position) / rb1
+        for j in range(grid.n_pairs):
+            p, q = devs["pinion"], devs["wheel"]
+            ref[a, :, j, :] = (p.flank(tp[a, j], s1[:, j, :], grid.face) + p.pitch_offset(tp[a, j])
+                               - p.runout_offset(th1)[:, None]
+                               + q.flank(tw[a, j], pair.line_of_action_length - s1[:, j, :], grid.face)
+                               - q.pitch_offset(tw[a, j]) + q.runout_offset(th1 * rb1 / rb2)[:, None]
+                               + 2e-5 * grid.face)
+    assert (tw == 5).any()
+    assert np.max(np.abs(g - ref)) < 1e-18

@@ -145,10 +145,29 @@ def error_gaps(pair: PairGeometry, grid: ContactGrid, zone: Zone, deviations: di
         d = deviations.get(name)
         if d is None or d.is_zero:
             continue
-        out += d.flank(tooth[:, None, :, None], roll[None], z)
-        out += sign * d.pitch_offset(tooth)[:, None, :, None]
+        _add_tooth_terms(out, d, tooth, roll, grid.face, sign)
         if d.runout:
             out -= sign * d.runout_offset(angles[name])[:, :, None, None]
     if slope:
         out += slope * z
     return out
+
+
+def _add_tooth_terms(out: NDArray[np.float64], d: ToothDeviations, tooth: NDArray[np.intp], roll: NDArray[np.float64],
+                     face: NDArray[np.float64], sign: float) -> None:
+    """Add to ``out`` (M, n_pos, n_pairs, n_s) the flank deviations of each mesh's teeth ``tooth`` (M, n_pairs) at
+    the rolls ``roll`` (n_pos, n_pairs, n_s) and face positions ``face`` (n_s,), and ``sign`` times their pitch
+    offsets: :meth:`ToothDeviations.flank` + :meth:`ToothDeviations.pitch_offset`, written as the per-tooth
+    coefficients of the shape functions ``u, 4u^2, v, 4v^2, 1`` (the same for every tooth) times those
+    functions, one matrix product per grid pair; the measured topographies on the meshes of their teeth."""
+    u = (roll - d.roll_mid) / d.roll_range
+    v = np.broadcast_to(face / d.face_width, u.shape)
+    basis = np.stack([u, 4.0 * u * u, v, 4.0 * v * v, np.ones_like(u)])            # (5, n_pos, n_pairs, n_s)
+    coef = np.stack([d.profile_slope, d.profile_form, d.helix_slope, d.helix_form,
+                     sign * d.pitch_offset(np.arange(d.teeth))], axis=1)[tooth]     # (M, n_pairs, 5)
+    M, (n_pos, n_pairs, n_s) = tooth.shape[0], u.shape
+    for j in range(n_pairs):
+        out[:, :, j, :] += (coef[:, j, :] @ basis[:, :, j, :].reshape(5, n_pos * n_s)).reshape(M, n_pos, n_s)
+    for t, table in d.topography.items():
+        for m, j in zip(*np.nonzero(tooth == t)):
+            out[m, :, j, :] += table(roll[:, j, :], np.broadcast_to(face, (n_pos, n_s)))

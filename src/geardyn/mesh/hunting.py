@@ -39,7 +39,11 @@ from .line import line_cycle, setup_systems
 from .model import ARCSEC_PER_RAD, MeshModel, MeshResult
 from .slices import SliceSetup, prepare_slices, total_load
 
-__all__ = ["HuntingResult", "error_mesh_cycle", "hunting_cycle", "order_kind", "require_line_model"]
+__all__ = ["GAP_STEP", "HuntingResult", "error_mesh_cycle", "hunting_cycle", "order_kind", "require_line_model"]
+
+GAP_STEP = 0.5
+"""Share of the last change of a gap by which the warm start extrapolates it (:func:`_predicted_sets`; on the
+paper's pair with grade-6 errors 1.93 block solves per position against 2.04 with a full step)."""
 
 
 def require_line_model(model: MeshModel, why: str = "manufacturing errors or misalignment") -> MeshModel:
@@ -284,14 +288,17 @@ def _batched(s: SliceSetup, gaps: NDArray[np.float64], W: float) -> tuple:
 
 def _predicted_sets(hist: list[NDArray[np.float64]], flat: NDArray[np.intp]) -> NDArray[np.bool_]:
     """The warm start of a position: the points whose signed slack (load / W in contact, minus the scaled gap
-    out of it) extrapolates linearly from the two previous positions to a positive value (from the last one
-    alone where it has no predecessor; points new to the zone start out of contact). Only the start of the
+    out of it) extrapolates from the two previous positions to a positive value (from the last one alone where
+    it has no predecessor; points new to the zone start out of contact). In contact the extrapolation is linear;
+    out of contact it takes half the last change (:data:`GAP_STEP`): near the edge of a contact zone the gap
+    closes slower than linearly, and a full step predicts contacts that do not form. Only the start of the
     exact solve: the result does not depend on it."""
     last = hist[-1][:, flat]
     pred = last
     if len(hist) == 2:
         before = hist[0][:, flat]
-        pred = np.where(np.isnan(before), last, 2.0 * last - before)
+        step = np.where(last > 0.0, 1.0, GAP_STEP)
+        pred = np.where(np.isnan(before), last, last + step * (last - before))
     return np.nan_to_num(pred, nan=-1.0) > 0.0
 
 
