@@ -23,7 +23,8 @@ mesh's small system has only its own points out of contact beyond them, ``I \ I0
 are the columns of one matrix product with ``H0``. The contact sets of the meshes differ (with ISO
 grade-6 errors 60-120 distinct sets among the 147 meshes of a position), so a factorisation per
 distinct set would not be shared much; the base set is what they do share. Each mesh's set is updated by block pivoting: all points with a negative load are
-dropped at once; when none is negative, all inactive points with a negative gap are added at once. A
+dropped and all inactive points with a negative gap (at the loads clipped to zero) are added at once
+(after :data:`SIMULTANEOUS_ROUNDS` rounds the gaps only once no load is negative). A
 mesh is done when the KKT conditions hold to the tolerance of the exact solver (loads ``>= -tol W``,
 gaps ``>= -tol scale``, ``scale = max(C_kk) W + spread(e)``): the solution of this strictly convex
 problem is unique, so it is the exact solver's. A mesh whose sets cycle is handed to the exact
@@ -47,6 +48,10 @@ _BUCKETS = (0, 8, 16, 32, 64, 128, 256, 512, 1 << 30)
 
 MAX_ROUNDS = 30
 """Block-pivoting rounds before a mesh is handed to the exact active-set solver."""
+
+SIMULTANEOUS_ROUNDS = 5
+"""Rounds in which a mesh drops its negative loads and adds its violated gaps at once; after them the gaps are
+added only once no load is negative (the slower rule that cycles less)."""
 
 
 @dataclass(frozen=True)
@@ -245,7 +250,7 @@ def solve_batch(C: NDArray[np.float64], E: NDArray[np.float64], W: float, candid
     F, delta, tangent = np.zeros((M, n)), np.zeros(M), np.zeros(M)
     rounds = np.zeros(M, dtype=np.int64)
     done = np.zeros(M, dtype=bool)
-    for _ in range(max_rounds):
+    for r in range(max_rounds):
         todo = np.flatnonzero(~done)
         if todo.size == 0:
             break
@@ -256,17 +261,18 @@ def solve_batch(C: NDArray[np.float64], E: NDArray[np.float64], W: float, candid
         rounds[todo] += 1
         neg = (Ft < -tol * W) & S
         bad = neg.any(axis=1)
-        S[bad] &= ~neg[bad]
-        ok = np.flatnonzero(~bad)
-        Fo = np.maximum(Ft[ok], 0.0)
-        g = Fo @ C + E[todo[ok]] - dt[ok, None]
-        viol = (g < -tol * scale[todo[ok], None]) & ~S[ok]
+        Fo = np.maximum(Ft, 0.0)
+        g = Fo @ C + E[todo] - dt[:, None]
+        viol = (g < -tol * scale[todo, None]) & ~S
+        if r >= SIMULTANEOUS_ROUNDS:
+            viol[bad] = False
         more = viol.any(axis=1)
-        S[ok[more]] |= viol[more]
+        S &= ~neg
+        S |= viol
         A[todo] = S
-        fin = ok[~more]
+        fin = np.flatnonzero(~bad & ~more)
         m = todo[fin]
-        F[m], delta[m], tangent[m], done[m] = Fo[~more], dt[fin], su[fin], True
+        F[m], delta[m], tangent[m], done[m] = Fo[fin], dt[fin], su[fin], True
         zero = m[((F[m] <= 0.0) & A[m]).any(axis=1)]            # a point of the set at exactly zero load
         if zero.size:
             tangent[zero] = _loads(C, H, F[zero] > 0.0, E[zero], W)[2]

@@ -39,11 +39,7 @@ from .line import line_cycle, setup_systems
 from .model import ARCSEC_PER_RAD, MeshModel, MeshResult
 from .slices import SliceSetup, prepare_slices, total_load
 
-__all__ = ["GAP_STEP", "HuntingResult", "error_mesh_cycle", "hunting_cycle", "order_kind", "require_line_model"]
-
-GAP_STEP = 0.5
-"""Share of the last change of a gap by which the warm start extrapolates it (:func:`_predicted_sets`; on the
-paper's pair with grade-6 errors 1.93 block solves per position against 2.04 with a full step)."""
+__all__ = ["HuntingResult", "error_mesh_cycle", "hunting_cycle", "order_kind", "require_line_model"]
 
 
 def require_line_model(model: MeshModel, why: str = "manufacturing errors or misalignment") -> MeshModel:
@@ -270,36 +266,36 @@ def _batched(s: SliceSetup, gaps: NDArray[np.float64], W: float) -> tuple:
     it = np.zeros((M, n_pos), np.int64)
     fallback = 0
     sy = setup_systems(s)
-    hist: list[NDArray[np.float64]] = []                  # signed slack of the last two positions (M, n_flat)
-    for i in range(n_pos):
+    hist: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []   # (loads (M, n_flat), approach (M,)) of the
+    for i in range(n_pos):                                              # last two positions
         jj, kk, flat, C = sy.pair[i], sy.slice[i], sy.flat[i], sy.matrix[i]
         E = gaps[:, i, jj, kk]
-        cand = _predicted_sets(hist, flat) if i else np.ones((M, flat.size), bool)
+        cand = _predicted_sets(hist, flat, C, E) if i else np.ones((M, flat.size), bool)
         sol = solve_batch(C, E, W, cand, inverse=sy.inverse(i))
         loads[:, i, jj, kk] = sol.loads
         lte[:, i], nlte[:, i], k_t[:, i], it[:, i] = sol.approach, E.min(axis=1), sol.tangent, sol.rounds
         fallback += sol.fallback
-        slack = np.full((M, n_pairs * n_s), np.nan)
-        g = sol.loads @ C + E - sol.approach[:, None]
-        slack[:, flat] = np.where(sol.loads > 0.0, sol.loads / W, -g / sol.scale[:, None])
-        hist = [hist[-1], slack] if hist else [slack]
+        F = np.zeros((M, n_pairs * n_s))
+        F[:, flat] = sol.loads
+        hist = [hist[-1], (F, sol.approach)] if hist else [(F, sol.approach)]
     return lte, nlte, k_t, loads, it, fallback
 
 
-def _predicted_sets(hist: list[NDArray[np.float64]], flat: NDArray[np.intp]) -> NDArray[np.bool_]:
-    """The warm start of a position: the points whose signed slack (load / W in contact, minus the scaled gap
-    out of it) extrapolates from the two previous positions to a positive value (from the last one alone where
-    it has no predecessor; points new to the zone start out of contact). In contact the extrapolation is linear;
-    out of contact it takes half the last change (:data:`GAP_STEP`): near the edge of a contact zone the gap
-    closes slower than linearly, and a full step predicts contacts that do not form. Only the start of the
-    exact solve: the result does not depend on it."""
-    last = hist[-1][:, flat]
-    pred = last
+def _predicted_sets(hist: list[tuple[NDArray[np.float64], NDArray[np.float64]]], flat: NDArray[np.intp],
+                    C: NDArray[np.float64], E: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """The warm start of a position: the loads and the approach extrapolated linearly from the two previous
+    positions (from the last one alone after the first), ``F* = 2 F_-1 - F_-2``, ``delta* = 2 delta_-1 -
+    delta_-2``; a point is in the set where ``F* > 0`` or, for the others, where the gap that these loads give
+    at this position, ``C max(F*, 0) + e - delta*``, is negative (points new to the zone: no load, their gap
+    decides). Only the start of the exact solve: the result does not depend on it. On the paper's pair with
+    grade-6 errors this needs 1.43 block solves per mesh and position, against 1.93 when the signed slack
+    (load, or gap over its scale) is extrapolated instead, and 3.0 from the previous set plus the new points."""
+    F1, d1 = hist[-1][0][:, flat], hist[-1][1]
     if len(hist) == 2:
-        before = hist[0][:, flat]
-        step = np.where(last > 0.0, 1.0, GAP_STEP)
-        pred = np.where(np.isnan(before), last, last + step * (last - before))
-    return np.nan_to_num(pred, nan=-1.0) > 0.0
+        F0, d0 = hist[0][0][:, flat], hist[0][1]
+        F1, d1 = 2.0 * F1 - F0, 2.0 * d1 - d0
+    g = np.maximum(F1, 0.0) @ C + E - d1[:, None]
+    return (F1 > 0.0) | (g < 0.0)
 
 
 def _per_mesh(pair: PairGeometry, mods: dict[str, Modification], torque: float, model: MeshModel, s: SliceSetup,
