@@ -9,8 +9,8 @@ each position the compliance matrix of its points, the same in every mesh; only 
 (:func:`~geardyn.mesh.error_gaps.error_gaps`), and all meshes of a position are solved together,
 sharing the inverse of the position's compliance (:meth:`geardyn.mesh.systems.PositionSystems.inverse`)
 and its Schur complement on the points out of contact in every mesh
-(:func:`geardyn.mesh.batched.solve_batch`), each mesh warm-started from the contact set extrapolated
-from its two previous positions.
+(:func:`geardyn.mesh.batched.solve_batch`), each mesh warm-started from the contact set that its loads
+and approach, extrapolated from its two previous positions, give at the position (:func:`_predicted_sets`).
 With the load-dependent Hertz law every mesh is a line cycle of its own
 (:func:`geardyn.mesh.line_cycle` with the gaps of the mesh).
 
