@@ -182,7 +182,7 @@ def test_measured_topography_of_one_tooth(spur):
 def test_error_gaps_equal_the_tooth_deviations_point_by_point(pair, setup):
     """The gaps of :func:`error_gaps` (per-tooth coefficients times shape functions, one matrix product per grid
     pair) equal the deviations evaluated point by point with ``ToothDeviations.flank`` and ``pitch_offset``
-    and the runouts, for grade-5 errors on both gears, a runout and a measured (non-uniform) topography."""
+    and the runouts, for grade-5 errors and a runout on both gears and a measured (non-uniform) topography."""
     from geardyn.gear import Topography, ToothTopography
     from geardyn.mesh import error_gaps
     from geardyn.mesh.error_gaps import tooth_pairs
@@ -191,7 +191,8 @@ def test_error_gaps_equal_the_tooth_deviations_point_by_point(pair, setup):
     rr = np.array([w.start_active_roll - 1e-3, w.end_active_roll + 1e-3])
     topo = Topography(rr, np.array([-0.03, 0.03]), np.array([[0.0, 1e-6], [3e-6, -2e-6]]))
     devs = {"pinion": realise(GearErrors(accuracy_grade=5, seed=3, runout=4e-6, runout_phase=0.3), pair.pinion, 0),
-            "wheel": realise(GearErrors(accuracy_grade=5, seed=4, topography=(ToothTopography(5, topo),)), w, 1)}
+            "wheel": realise(GearErrors(accuracy_grade=5, seed=4, runout=3e-6, runout_phase=-1.1,
+                                       topography=(ToothTopography(5, topo),)), w, 1)}
     meshes = np.array([0, 3, 5, 6, 40, 146])
     g = error_gaps(pair, setup.grid, setup.zone, devs, 2e-5, meshes)
     grid, s1 = setup.grid, setup.zone.roll

@@ -134,40 +134,59 @@ def error_gaps(pair: PairGeometry, grid: ContactGrid, zone: Zone, deviations: di
     """
     meshes = np.asarray(meshes, dtype=np.intp)
     n_pos, n_pairs, n_s = grid.pinion_roll.shape
+    M = meshes.size
     tp, tw = tooth_pairs(pair, meshes, n_pairs)
-    out = np.zeros((meshes.size, n_pos, n_pairs, n_s))
     s1 = zone.roll
     rolls = {"pinion": (s1, tp, 1.0), "wheel": (pair.line_of_action_length - s1, tw, -1.0)}
-    theta1 = (meshes[:, None] * grid.base_pitch + grid.mesh_position[None, :]) / pair.pinion.base_radius
-    angles = {"pinion": theta1, "wheel": theta1 * pair.pinion.base_radius / pair.wheel.base_radius}
-    z = grid.face[None, None, None, :]
+    coefs, bases, tables = [], [], []
     for name, (roll, tooth, sign) in rolls.items():
         d = deviations.get(name)
         if d is None or d.is_zero:
             continue
-        _add_tooth_terms(out, d, tooth, roll, grid.face, sign)
+        c, b = _tooth_terms(d, tooth, roll, grid.face, sign)
+        coefs.append(c)
+        bases.append(b)
         if d.runout:
-            out -= sign * d.runout_offset(angles[name])[:, :, None, None]
+            c, b = _runout_terms(grid, d, meshes, sign, getattr(pair, name).base_radius)
+            coefs.append(np.broadcast_to(c, (M, n_pairs, 2)))
+            bases.append(np.broadcast_to(b, (2, n_pos, n_pairs, n_s)))
+        tables += [(t, table, tooth, roll) for t, table in d.topography.items()]
     if slope:
-        out += slope * z
+        coefs.append(np.full((M, n_pairs, 1), float(slope)))
+        bases.append(np.broadcast_to(grid.face, (1, n_pos, n_pairs, n_s)))
+    out = np.zeros((M, n_pos, n_pairs, n_s))
+    if coefs:                                  # every term: a coefficient per mesh and pair times a shape
+        c, b = np.concatenate(coefs, axis=2), np.concatenate(bases, axis=0)
+        K = c.shape[2]
+        prod = c.transpose(1, 0, 2) @ b.transpose(2, 0, 1, 3).reshape(n_pairs, K, n_pos * n_s)
+        out[...] = prod.reshape(n_pairs, M, n_pos, n_s).transpose(1, 2, 0, 3)
+    for t, table, tooth, roll in tables:
+        for m, j in zip(*np.nonzero(tooth == t)):
+            out[m, :, j, :] += table(roll[:, j, :], np.broadcast_to(grid.face, (n_pos, n_s)))
     return out
 
 
-def _add_tooth_terms(out: NDArray[np.float64], d: ToothDeviations, tooth: NDArray[np.intp], roll: NDArray[np.float64],
-                     face: NDArray[np.float64], sign: float) -> None:
-    """Add to ``out`` (M, n_pos, n_pairs, n_s) the flank deviations of each mesh's teeth ``tooth`` (M, n_pairs) at
-    the rolls ``roll`` (n_pos, n_pairs, n_s) and face positions ``face`` (n_s,), and ``sign`` times their pitch
-    offsets: :meth:`ToothDeviations.flank` + :meth:`ToothDeviations.pitch_offset`, written as the per-tooth
-    coefficients of the shape functions ``u, 4u^2, v, 4v^2, 1`` (the same for every tooth) times those
-    functions, one matrix product per grid pair; the measured topographies on the meshes of their teeth."""
+def _tooth_terms(d: ToothDeviations, tooth: NDArray[np.intp], roll: NDArray[np.float64], face: NDArray[np.float64],
+                 sign: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(coefficients (M, n_pairs, 5), shapes (5, n_pos, n_pairs, n_s))`` of the flank deviations of each mesh's
+    teeth ``tooth`` (M, n_pairs) at the rolls ``roll`` (n_pos, n_pairs, n_s) and face positions ``face`` (n_s,),
+    and ``sign`` times their pitch offsets (:meth:`ToothDeviations.flank` without the topographies, plus
+    :meth:`ToothDeviations.pitch_offset`): the per-tooth coefficients of the shape functions ``u, 4u^2, v,
+    4v^2, 1``, the same for every tooth."""
     u = (roll - d.roll_mid) / d.roll_range
     v = np.broadcast_to(face / d.face_width, u.shape)
-    basis = np.stack([u, 4.0 * u * u, v, 4.0 * v * v, np.ones_like(u)])            # (5, n_pos, n_pairs, n_s)
+    basis = np.stack([u, 4.0 * u * u, v, 4.0 * v * v, np.ones_like(u)])
     coef = np.stack([d.profile_slope, d.profile_form, d.helix_slope, d.helix_form,
-                     sign * d.pitch_offset(np.arange(d.teeth))], axis=1)[tooth]     # (M, n_pairs, 5)
-    M, (n_pos, n_pairs, n_s) = tooth.shape[0], u.shape
-    for j in range(n_pairs):
-        out[:, :, j, :] += (coef[:, j, :] @ basis[:, :, j, :].reshape(5, n_pos * n_s)).reshape(M, n_pos, n_s)
-    for t, table in d.topography.items():
-        for m, j in zip(*np.nonzero(tooth == t)):
-            out[m, :, j, :] += table(roll[:, j, :], np.broadcast_to(face, (n_pos, n_s)))
+                     sign * d.pitch_offset(np.arange(d.teeth))], axis=1)[tooth]
+    return coef, basis
+
+
+def _runout_terms(grid: ContactGrid, d: ToothDeviations, meshes: NDArray[np.intp], sign: float,
+                  rb: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``-sign e cos(theta + phase)`` with the gear's rotation ``theta = (m p_bt + mu) / r_b`` split as
+    ``cos(a_m) cos(b_mu) - sin(a_m) sin(b_mu)`` (``r_b`` = ``rb`` of the gear): coefficients (M, 1, 2) of the
+    mesh and shapes (2, n_pos, 1, 1) of the position (:meth:`ToothDeviations.runout_offset`)."""
+    a = meshes * grid.base_pitch / rb
+    b = grid.mesh_position / rb + d.runout_phase
+    coef = -sign * d.runout * np.stack([np.cos(a), -np.sin(a)], axis=1)[:, None, :]
+    return coef, np.stack([np.cos(b), np.sin(b)])[:, :, None, None]
