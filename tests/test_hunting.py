@@ -210,3 +210,26 @@ def test_error_gaps_equal_the_tooth_deviations_point_by_point(pair, setup):
                                + 2e-5 * grid.face)
     assert (tw == 5).any()
     assert np.max(np.abs(g - ref)) < 1e-18
+
+
+@pytest.mark.parametrize("simultaneous", [0, 2, 30])
+def test_batch_solver_pivoting_rules_from_random_starts(monkeypatch, simultaneous):
+    """From random start sets (points to drop and to add in the same round) the block pivoting gives the exact
+    active-set solution whether it drops and adds at once in no round, the first two or all rounds
+    (``SIMULTANEOUS_ROUNDS``), and the rows that both rules handle end on the exact solver's contact sets."""
+    import geardyn.mesh.batched as batched
+
+    monkeypatch.setattr(batched, "SIMULTANEOUS_ROUNDS", simultaneous)
+    rng = np.random.default_rng(5)
+    n, M, W = 24, 60, 4e3
+    B = rng.normal(size=(n, n))
+    C = (B @ B.T + n * np.eye(n)) * 1e-10
+    E = rng.uniform(0.0, 3e-6, size=(M, n))
+    start = rng.random((M, n)) < 0.5
+    sol = solve_batch(C, E, W, start)
+    assert sol.rounds.max() > 2
+    for m in range(M):
+        ref = solve_load_distribution(C, E[m], W)
+        assert np.max(np.abs(sol.loads[m] - ref.loads)) <= 1e-9 * W
+        assert sol.approach[m] == pytest.approx(ref.approach, rel=1e-12)
+        assert np.array_equal(sol.loads[m] > 0, ref.loads > 0)
