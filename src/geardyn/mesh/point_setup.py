@@ -106,26 +106,31 @@ class PositionLaws:
     cont: dict[int, LinePair]
 
 
-_LAWS: dict[int, tuple[Any, tuple, NominalPoints, list[PositionLaws]]] = {}
+_LAWS: dict[int, tuple[Any, Any, tuple, NDArray[np.float64], NominalPoints, list[PositionLaws]]] = {}
 _LAWS_MEMORY = 4
 
 
 def cycle_laws(st: PointSetting, mods: dict[str, Modification]) -> tuple[NominalPoints, list[PositionLaws]]:
     """Nominal points and pair laws of every position (torque independent): kept for the last
-    :data:`_LAWS_MEMORY` setups, so that the torques of a Harris map (one setup) share them."""
+    :data:`_LAWS_MEMORY` compliance parts (the arrays :func:`geardyn.mesh.slices.prepare_slices`
+    shares between the setups of one pair and model), recognised by those arrays (same objects), the
+    modifications, the compliance scale, the reference depth and equal gaps; so the torques of a
+    Harris map and repeated cycles of one pair and modifications share them."""
     s = st.slices
     try:
         key = (st.compliance_scale, st.kappa, tuple(sorted(mods.items())))
         hash(key)
     except TypeError:
         key = None
-    hit = _LAWS.get(id(s)) if key is not None else None
-    if hit is not None and hit[0]() is s and hit[1] == key:
-        return hit[2], hit[3]
+    hit = _LAWS.get(id(s.C_pair)) if key is not None else None
+    if (hit is not None and hit[0]() is s.C_pair and hit[1]() is s.zone.fraction and hit[2] == key
+            and np.array_equal(hit[3], s.gaps)):
+        return hit[4], hit[5]
     pts = nominal_points(st, mods)
     laws = [position_laws(i, st, pts) for i in range(s.grid.pinion_roll.shape[0])]
     if key is not None:
-        _LAWS[id(s)] = (weakref.ref(s), key, pts, laws)
+        _LAWS.pop(id(s.C_pair), None)
+        _LAWS[id(s.C_pair)] = (weakref.ref(s.C_pair), weakref.ref(s.zone.fraction), key, s.gaps.copy(), pts, laws)
         while len(_LAWS) > _LAWS_MEMORY:
             _LAWS.pop(next(iter(_LAWS)))
     return pts, laws
