@@ -40,7 +40,6 @@ from ..gear import Modification, PairGeometry
 from .line import PositionCoupling, WarmStart, setup_systems, solve_position
 from .model import MeshModel, MeshResult
 from .point_coupled import coupled_common_approach, coupled_slice_loads, coupled_tangent
-from .point_batched import BatchedPositions, BatchedSolution, batched_positions, solve_batched
 from .point_newton import NewtonPosition, PositionProblem, solve_point_position
 from .point_pairs import LinePair, PointPair, point_pair, solve_common_approach
 from .point_setup import NominalPoints, PointSetting, PositionLaws, cycle_laws, nominal_points, point_setting
@@ -125,7 +124,6 @@ class _CycleState:
     det: dict[str, NDArray[np.float64]]
     worst: tuple[float, float, float] | None = None
     warm: WarmStart | None = None          # warm start of the line-only positions
-    fallback: int = 0                      # positions left to the sequential solver by the batched one
 
     @classmethod
     def empty(cls, n_pos: int, n_pairs: int, n_s: int) -> _CycleState:
@@ -196,10 +194,9 @@ def point_contact_cycle(pair: PairGeometry, mods: dict[str, Modification] | None
     pts, laws = cycle_laws(st, mods)
     n_pos, n_pairs, n_s = s.grid.pinion_roll.shape
     state = _CycleState.empty(n_pos, n_pairs, n_s)
-    pairs = [_position_pairs(i, st, pts, laws[i], state) for i in range(n_pos)]
-    batch = _batched(st, laws, pairs)
-    for i, (point, line) in enumerate(pairs):
-        _solve_and_record(i, point, line, st, state, batch)
+    for i in range(n_pos):
+        point, line = _position_pairs(i, st, pts, laws[i], state)
+        _solve_and_record(i, point, line, st, state)
     if warn:
         _warn_cycle(st, state)
     res = MeshResult(pair=pair, grid=s.grid, fraction=s.zone.fraction, torque=float(torque), total_load=W,
@@ -261,52 +258,9 @@ def _position_pairs(i: int, st: PointSetting, pts: NominalPoints, laws: Position
     return laws.point, laws.line
 
 
-def _batched(st: PointSetting, laws: list[PositionLaws], pairs: list[tuple[dict[int, PointPair], dict[int, LinePair]]]
-             ) -> tuple[dict[int, int], BatchedSolution] | None:
-    """The Newton solution of all positions with a point pair at once (:mod:`geardyn.mesh.point_batched`;
-    the padded arrays kept with the torque-independent laws): ``({position: row}, solution)``."""
-    with_point = [i for i, (point, _) in enumerate(pairs) if point]
-    if not with_point:
-        return None
-    hit = _BATCHES.get(id(laws))
-    if hit is None or hit[0] is not laws:
-        bp = batched_positions([(i, _problem(i, pairs[i][0], st)) for i in with_point], st.slices.grid.n_pairs)
-        _BATCHES[id(laws)] = (laws, bp)
-        while len(_BATCHES) > 4:
-            _BATCHES.pop(next(iter(_BATCHES)))
-    else:
-        bp = hit[1]
-    cont = np.zeros(bp.has_pp.shape, dtype=bool)
-    shift = np.full(bp.has_pp.shape, np.nan)             # offsets of the continued line laws, when first needed
-    for b, point in enumerate(bp.point):
-        for j, pp in point.items():
-            cont[b, j] = pp.cont is not None
-    return {int(i): b for b, i in enumerate(bp.pos)}, solve_batched(bp, st.W, cont, shift)
-
-
-_BATCHES: dict[int, tuple[list[PositionLaws], BatchedPositions]] = {}
-
-
-def _from_batch(i: int, point: dict[int, PointPair], st: PointSetting,
-                batch: tuple[dict[int, int], BatchedSolution] | None) -> NewtonPosition | None:
-    """Position ``i`` of the batched solution (None: not converged there)."""
-    if batch is None or i not in batch[0]:
-        return None
-    b, sol = batch[0][i], batch[1]
-    if not sol.ok[b]:
-        return None
-    jj = setup_systems(st.slices).pair[i]
-    return NewtonPosition(delta=float(sol.delta[b]), loads=sol.loads[b, :jj.size].copy(),
-                          w_pairs={int(j): float(sol.w_pairs[b, j]) for j in np.unique(jj)},
-                          beyond={j: bool(sol.beyond[b, j]) for j in point}, tangent=float(sol.tangent[b]),
-                          iterations=int(sol.iterations[b]))
-
-
 def _solve_and_record(i: int, point: dict[int, PointPair], line: dict[int, LinePair], st: PointSetting,
-                      state: _CycleState, batch: tuple[dict[int, int], BatchedSolution] | None = None) -> None:
-    """Common approach of position ``i`` and the loads, tangent stiffness and diagnostics it gives
-    (from the batched solution where it converged, else the sequential Newton solution, else the
-    fixed point)."""
+                      state: _CycleState) -> None:
+    """Common approach of position ``i`` and the loads, tangent stiffness and diagnostics it gives."""
     s = st.slices
     cross = None if s.cross is None else PositionCoupling(s.cross.scaled(st.compliance_scale), i)
     if not point:
@@ -317,10 +271,7 @@ def _solve_and_record(i: int, point: dict[int, PointPair], line: dict[int, LineP
         state.loads[i, jj, kk] = sol.loads
         delta, n_eval, kt = sol.approach, sol.iterations, sol.tangent
     else:
-        nw = _from_batch(i, point, st, batch)
-        if nw is None:
-            state.fallback += 1
-            nw = solve_point_position(_problem(i, point, st), _previous_loads(i, point, line, state, st.W, True))
+        nw = solve_point_position(_problem(i, point, st), _previous_loads(i, point, line, state, st.W, True))
         if nw is not None:
             state.loads[i][s.zone.mask[i]] = nw.loads
             _record_newton(i, point, nw, state, float(s.grid.pinion_angle[i]))
