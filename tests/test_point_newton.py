@@ -85,3 +85,32 @@ def test_harris_map_shares_the_torque_independent_pair_laws(pair):
         for k, t in enumerate(torques):
             r = point_contact_cycle(pair, MODS, float(t), model, setup=replace(setup))
             assert hm.lte_pp[k] == np.ptp(r.lte) and hm.stiffness_mean[k] == r.mesh_stiffness.mean()
+
+
+def test_kept_laws_and_problems_give_the_cold_results(pair):
+    """Repeated cycles with fresh setups of the same pair and modifications reuse the kept pair laws
+    and position problems (geardyn.mesh.point_setup.cycle_laws, recognised by the shared compliance
+    arrays and equal gaps): bit-identical to a cycle with the memories cleared; a setup with other
+    gaps (same modifications) is not mistaken for them."""
+    from dataclasses import replace
+
+    import geardyn.mesh.point_setup as setup_module
+    from geardyn.mesh import prepare_slices
+
+    def cold(setup, torque):
+        setup_module._LAWS.clear()
+        point_module._PROBLEMS.clear()
+        return point_contact_cycle(pair, MODS, torque, SMALL, setup=setup, warn=False)
+
+    for torque in (300.0, 2000.0):
+        ref = cold(prepare_slices(pair, MODS, SMALL), torque)
+        for _ in range(2):
+            r = point_contact_cycle(pair, MODS, torque, SMALL, setup=prepare_slices(pair, MODS, SMALL), warn=False)
+            assert np.array_equal(r.lte, ref.lte) and np.array_equal(r.loads, ref.loads)
+            assert np.array_equal(r.tangent_stiffness, ref.tangent_stiffness)
+    s = prepare_slices(pair, MODS, SMALL)
+    shifted = replace(s, gaps=s.gaps + 2e-6 * (s.grid.face / s.grid.face.max())[None, None, :] ** 2)
+    r = point_contact_cycle(pair, MODS, 1000.0, SMALL, setup=shifted, warn=False)
+    ref = cold(shifted, 1000.0)
+    assert np.array_equal(r.lte, ref.lte) and np.array_equal(r.loads, ref.loads)
+    assert not np.allclose(r.lte, point_contact_cycle(pair, MODS, 1000.0, SMALL, setup=s, warn=False).lte, rtol=1e-6)

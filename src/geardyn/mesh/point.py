@@ -196,7 +196,7 @@ def point_contact_cycle(pair: PairGeometry, mods: dict[str, Modification] | None
     state = _CycleState.empty(n_pos, n_pairs, n_s)
     for i in range(n_pos):
         point, line = _position_pairs(i, st, pts, laws[i], state)
-        _solve_and_record(i, point, line, st, state)
+        _solve_and_record(i, point, line, st, state, laws[i])
     if warn:
         _warn_cycle(st, state)
     res = MeshResult(pair=pair, grid=s.grid, fraction=s.zone.fraction, torque=float(torque), total_load=W,
@@ -259,7 +259,7 @@ def _position_pairs(i: int, st: PointSetting, pts: NominalPoints, laws: Position
 
 
 def _solve_and_record(i: int, point: dict[int, PointPair], line: dict[int, LinePair], st: PointSetting,
-                      state: _CycleState) -> None:
+                      state: _CycleState, laws: PositionLaws | None = None) -> None:
     """Common approach of position ``i`` and the loads, tangent stiffness and diagnostics it gives."""
     s = st.slices
     cross = None if s.cross is None else PositionCoupling(s.cross.scaled(st.compliance_scale), i)
@@ -271,7 +271,7 @@ def _solve_and_record(i: int, point: dict[int, PointPair], line: dict[int, LineP
         state.loads[i, jj, kk] = sol.loads
         delta, n_eval, kt = sol.approach, sol.iterations, sol.tangent
     else:
-        nw = solve_point_position(_problem(i, point, st), _previous_loads(i, point, line, state, st.W, True))
+        nw = solve_point_position(_problem(i, point, st, laws), _previous_loads(i, point, line, state, st.W, True))
         if nw is not None:
             state.loads[i][s.zone.mask[i]] = nw.loads
             _record_newton(i, point, nw, state, float(s.grid.pinion_angle[i]))
@@ -285,8 +285,13 @@ def _solve_and_record(i: int, point: dict[int, PointPair], line: dict[int, LineP
     state.k_tan[i] = kt
 
 
-def _problem(i: int, point: dict[int, PointPair], st: PointSetting) -> PositionProblem:
-    """Position ``i`` as the Newton problem of :mod:`geardyn.mesh.point_newton`."""
+def _problem(i: int, point: dict[int, PointPair], st: PointSetting, laws: PositionLaws | None = None) -> PositionProblem:
+    """Position ``i`` as the Newton problem of :mod:`geardyn.mesh.point_newton` (its torque-independent
+    arrays kept with the position's laws ``laws`` when given, for the next torque or cycle)."""
+    hit = _PROBLEMS.get(id(laws)) if laws is not None else None
+    if hit is not None and hit[0] is laws:
+        M, e, c_h, rows = hit[1]
+        return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W)
     s = st.slices
     sy = setup_systems(s)
     jj, kk = sy.pair[i], sy.slice[i]
@@ -299,7 +304,17 @@ def _problem(i: int, point: dict[int, PointPair], st: PointSetting) -> PositionP
     starts = np.concatenate([[0], cuts])
     stops = np.concatenate([cuts, [jj.size]])
     rows = {int(jj[a]): slice(int(a), int(b)) for a, b in zip(starts, stops)}
-    return PositionProblem(M=M, e=s.gaps[i, jj, kk], c_h=c_h, rows=rows, point=point, W=st.W)
+    e = s.gaps[i, jj, kk]
+    if laws is not None:
+        _PROBLEMS[id(laws)] = (laws, (M, e, c_h, rows))
+        while len(_PROBLEMS) > _PROBLEMS_MEMORY:
+            _PROBLEMS.pop(next(iter(_PROBLEMS)))
+    return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W)
+
+
+_PROBLEMS: dict[int, tuple[PositionLaws, tuple]] = {}
+_PROBLEMS_MEMORY = 1024
+"""Positions whose problem arrays are kept (with the laws of :func:`point_setup.cycle_laws`)."""
 
 
 def _record_newton(i: int, point: dict[int, PointPair], nw: NewtonPosition, state: _CycleState,

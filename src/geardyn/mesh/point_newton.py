@@ -120,7 +120,7 @@ def _shape(pp: PointPair, w: float) -> tuple[NDArray[np.float64], NDArray[np.flo
     c = pp.ext1 * w ** (1.0 / 3.0)
     lo = np.minimum(np.maximum(pp.xi_lo / c, -1.0), 1.0)
     hi = np.minimum(np.maximum(pp.xi_hi / c, -1.0), 1.0)
-    g = (hi - lo) - (hi**3 - lo**3) / 3.0
+    g = (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.0
     q = lo * (1.0 - lo * lo) - hi * (1.0 - hi * hi)     # c dg/dc (0 where clipped)
     gs = g.sum()
     f = g / gs
