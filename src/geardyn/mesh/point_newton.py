@@ -170,7 +170,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
     W, M, e, c_h = prob.W, prob.M, prob.e, prob.c_h
     n = e.size
     branch, d, F, active = _start(prob, start)
-    diag = float(np.max(np.diagonal(M)))
+    diag = float(M.diagonal().max())
     tol_g = 1e-12 * diag * W
     n_cache: dict[tuple[int, ...], NDArray[np.float64]] = {}
     for it in range(1, MAX_STEPS + 1):
@@ -194,7 +194,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
                 N[k, k] -= c_h[k]
             n_cache[key] = N
         NF = N @ F
-        act_idx = np.flatnonzero(active)
+        act_idx = active.nonzero()[0]
         p = len(ell)
         m = p + act_idx.size
         Rw = np.empty((m, n))
@@ -206,6 +206,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
         Rw[p:] = N[act_idx]
         R[p:] = NF[act_idx] + e[act_idx]
         sj_of: dict[int, tuple[float, NDArray[np.float64]]] = {}
+        count = None
         for j, b in branch.items():
             if b != BEYOND:
                 continue
@@ -218,7 +219,9 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
             sig = NF[r] - t[r]
             sj = float(Fj @ sig) / S
             sj_of[j] = (sj, sig)
-            a, b = np.searchsorted(act_idx, (r.start, r.stop)) + p       # its rows (act_idx is sorted)
+            if count is None:
+                count = np.concatenate(([0], np.cumsum(active)))
+            a, b = p + int(count[r.start]), p + int(count[r.stop])    # its rows (act_idx is sorted)
             t /= S
             t[r] = (sig - sj) / S
             own = Rw[a:b, r] + t[r]
@@ -242,7 +245,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
         if info != 0:
             return None
         sol = both[:, 0]
-        step = float(np.max(np.abs(sol[p:m]), initial=0.0))
+        step = float(np.abs(sol[p:m]).max()) if m > p else 0.0
         for k, j in enumerate(ell):
             step = max(step, abs(1.5 * shapes[j][0] / d[j] * sol[k]))
         delta = float(sol[m])
