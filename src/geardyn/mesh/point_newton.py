@@ -117,11 +117,14 @@ class NewtonPosition:
 
 def _shape(pp: PointPair, w: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Load shape ``f`` at ``w > 0`` and ``w df/dW`` (exact; ``f`` as :meth:`PointPair.shape`)."""
-    c = pp.ext1 * w ** (1.0 / 3.0)
-    lo = np.minimum(np.maximum(pp.xi_lo / c, -1.0), 1.0)
-    hi = np.minimum(np.maximum(pp.xi_hi / c, -1.0), 1.0)
-    g = (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.0
-    q = lo * (1.0 - lo * lo) - hi * (1.0 - hi * hi)     # c dg/dc (0 where clipped)
+    x = pp.xi_ends * (1.0 / (pp.ext1 * w ** (1.0 / 3.0)))
+    np.clip(x, -1.0, 1.0, out=x)
+    x2 = x * x
+    u = x - x * x2 / 3.0                                # primitive of 1 - x^2
+    v = x - x * x2                                      # x (1 - x^2)
+    k = pp.idx.size
+    g = u[k:] - u[:k]
+    q = v[:k] - v[k:]                                   # c dg/dc (0 where clipped)
     gs = g.sum()
     f = g / gs
     return f, (q - f * q.sum()) / (3.0 * gs)            # W df/dW = (c/3) df/dc

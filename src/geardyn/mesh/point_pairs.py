@@ -47,8 +47,12 @@ class PointPair:
     w_max: float                   # largest load whose ellipse fits [N]
     available: float
     cont: LinePair | None = None  # line-model law of the same slices, beyond w_max
+    xi_ends: NDArray[np.float64] | None = None   # (xi_lo, xi_hi) stacked (2 n,), set in __post_init__
     delta_sw: float = math.inf     # approach at w_max [m]
     _shift: float | None = None
+
+    def __post_init__(self) -> None:
+        self.xi_ends = np.concatenate([self.xi_lo, self.xi_hi])
 
     def continue_with_line(self, lp: LinePair) -> None:
         """Beyond ``w_max`` the pair follows the line law, shifted to be continuous at ``w_max``."""
