@@ -29,7 +29,9 @@ the converged branch; no central difference). ``None`` when no consistent state 
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -77,7 +79,7 @@ class PositionProblem:
     point: dict[int, PointPair]
     W: float
 
-    @property
+    @cached_property
     def line_slices(self) -> NDArray[np.bool_]:
         """The points of the line pairs (the pairs without a point contact)."""
         out = np.zeros(self.e.size, dtype=bool)
@@ -209,7 +211,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
         Rw[p:] = N[act_idx]
         R[p:] = NF[act_idx] + e[act_idx]
         sj_of: dict[int, tuple[float, NDArray[np.float64]]] = {}
-        count = None
+        act_list = None
         for j, b in branch.items():
             if b != BEYOND:
                 continue
@@ -222,9 +224,9 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
             sig = NF[r] - t[r]
             sj = float(Fj @ sig) / S
             sj_of[j] = (sj, sig)
-            if count is None:
-                count = np.concatenate(([0], np.cumsum(active)))
-            a, b = p + int(count[r.start]), p + int(count[r.stop])    # its rows (act_idx is sorted)
+            if act_list is None:
+                act_list = act_idx.tolist()
+            a, b = p + bisect_left(act_list, r.start), p + bisect_left(act_list, r.stop)   # its rows (sorted)
             t /= S
             t[r] = (sig - sj) / S
             own = Rw[a:b, r] + t[r]
@@ -287,7 +289,7 @@ def _last_step(prob: PositionProblem, ell: list[int], shapes: dict, d: dict, F: 
     p = len(ell)
     new = F[act_idx] + step[p:]
     dj = [d[j] + float(step[k]) for k, j in enumerate(ell)]
-    if np.any(new <= 0.0) or any(x <= 0.0 for x in dj):
+    if (new <= 0.0).any() or any(x <= 0.0 for x in dj):
         return
     F[act_idx] = new
     for k, j in enumerate(ell):
