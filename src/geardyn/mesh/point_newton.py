@@ -49,6 +49,7 @@ EARLY_CHECK = 1e-5
 """Below this step (over W) the contact set and branches are checked before converging."""
 
 ZERO, ELLIPSE, BEYOND = 0, 1, 2
+_sum = np.add.reduce           # ndarray.sum without its Python wrapper (hot loop)
 
 
 @dataclass(frozen=True)
@@ -120,16 +121,16 @@ class NewtonPosition:
 def _shape(pp: PointPair, w: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Load shape ``f`` at ``w > 0`` and ``w df/dW`` (exact; ``f`` as :meth:`PointPair.shape`)."""
     x = pp.xi_ends * (1.0 / (pp.ext1 * w ** (1.0 / 3.0)))
-    np.clip(x, -1.0, 1.0, out=x)
+    np.minimum(np.maximum(x, -1.0, out=x), 1.0, out=x)
     x2 = x * x
     u = x - x * x2 / 3.0                                # primitive of 1 - x^2
     v = x - x * x2                                      # x (1 - x^2)
     k = pp.idx.size
     g = u[k:] - u[:k]
     q = v[:k] - v[k:]                                   # c dg/dc (0 where clipped)
-    gs = g.sum()
+    gs = _sum(g)
     f = g / gs
-    return f, (q - f * q.sum()) / (3.0 * gs)            # W df/dW = (c/3) df/dc
+    return f, (q - f * _sum(q)) / (3.0 * gs)            # W df/dW = (c/3) df/dc
 
 
 def _start(prob: PositionProblem, x: NDArray[np.float64] | None) -> tuple[dict, dict, NDArray, NDArray]:
@@ -217,7 +218,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
                 continue
             r = prob.rows[j]
             Fj = F[r]
-            S = float(Fj.sum())
+            S = float(_sum(Fj))
             if S <= 0.0:
                 return None
             t = Fj @ N[r]                        # N symmetric: its own block's part is t[r]
@@ -245,7 +246,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
             J[m, k] = dw
         rhs = np.zeros((m + 1, 2))           # the Newton step and the tangent's dDelta/dW
         rhs[:m, 0] = -R
-        rhs[m] = W - F.sum(), 1.0
+        rhs[m] = W - _sum(F), 1.0
         lu, piv, both, info = dgesv(J, rhs, overwrite_a=1, overwrite_b=1)
         if info != 0:
             return None
