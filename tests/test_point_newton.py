@@ -99,7 +99,6 @@ def test_kept_laws_and_problems_give_the_cold_results(pair):
 
     def cold(setup, torque):
         setup_module._LAWS.clear()
-        point_module._PROBLEMS.clear()
         return point_contact_cycle(pair, MODS, torque, SMALL, setup=setup, warn=False)
 
     for torque in (300.0, 2000.0):

@@ -288,9 +288,9 @@ def _solve_and_record(i: int, point: dict[int, PointPair], line: dict[int, LineP
 def _problem(i: int, point: dict[int, PointPair], st: PointSetting, laws: PositionLaws | None = None) -> PositionProblem:
     """Position ``i`` as the Newton problem of :mod:`geardyn.mesh.point_newton` (its torque-independent
     arrays kept with the position's laws ``laws`` when given, for the next torque or cycle)."""
-    hit = _PROBLEMS.get(id(laws)) if laws is not None else None
-    if hit is not None and hit[0] is laws:
-        M, e, c_h, rows = hit[1]
+    hit = laws.memo.get("problem") if laws is not None else None
+    if hit is not None:
+        M, e, c_h, rows = hit
         return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W)
     s = st.slices
     sy = setup_systems(s)
@@ -306,15 +306,8 @@ def _problem(i: int, point: dict[int, PointPair], st: PointSetting, laws: Positi
     rows = {int(jj[a]): slice(int(a), int(b)) for a, b in zip(starts, stops)}
     e = s.gaps[i, jj, kk]
     if laws is not None:
-        _PROBLEMS[id(laws)] = (laws, (M, e, c_h, rows))
-        while len(_PROBLEMS) > _PROBLEMS_MEMORY:
-            _PROBLEMS.pop(next(iter(_PROBLEMS)))
+        laws.memo["problem"] = (M, e, c_h, rows)
     return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W)
-
-
-_PROBLEMS: dict[int, tuple[PositionLaws, tuple]] = {}
-_PROBLEMS_MEMORY = 1024
-"""Positions whose problem arrays are kept (with the laws of :func:`point_setup.cycle_laws`)."""
 
 
 def _record_newton(i: int, point: dict[int, PointPair], nw: NewtonPosition, state: _CycleState,

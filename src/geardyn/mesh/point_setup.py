@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -99,11 +99,13 @@ def nominal_points(st: PointSetting, mods: dict[str, Modification]) -> NominalPo
 @dataclass(frozen=True)
 class PositionLaws:
     """Torque-independent pair laws of one position: ``point`` (with ``cont[j]``, the line law of
-    the same slices, continued beyond ``w_max``) and ``line``."""
+    the same slices, continued beyond ``w_max``) and ``line``; ``memo`` keeps what the cycle derives
+    from them once (the position's Newton problem arrays, :mod:`geardyn.mesh.point`)."""
 
     point: dict[int, PointPair]
     line: dict[int, LinePair]
     cont: dict[int, LinePair]
+    memo: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
 
 _LAWS: dict[int, tuple[Any, Any, tuple, NDArray[np.float64], NominalPoints, list[PositionLaws]]] = {}
