@@ -29,7 +29,9 @@ the converged branch; no central difference). ``None`` when no consistent state 
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -47,6 +49,7 @@ EARLY_CHECK = 1e-5
 """Below this step (over W) the contact set and branches are checked before converging."""
 
 ZERO, ELLIPSE, BEYOND = 0, 1, 2
+_sum = np.add.reduce           # ndarray.sum without its Python wrapper (hot loop)
 
 
 @dataclass(frozen=True)
@@ -77,7 +80,7 @@ class PositionProblem:
     point: dict[int, PointPair]
     W: float
 
-    @property
+    @cached_property
     def line_slices(self) -> NDArray[np.bool_]:
         """The points of the line pairs (the pairs without a point contact)."""
         out = np.zeros(self.e.size, dtype=bool)
@@ -117,14 +120,17 @@ class NewtonPosition:
 
 def _shape(pp: PointPair, w: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Load shape ``f`` at ``w > 0`` and ``w df/dW`` (exact; ``f`` as :meth:`PointPair.shape`)."""
-    c = pp.ext1 * w ** (1.0 / 3.0)
-    lo = np.minimum(np.maximum(pp.xi_lo / c, -1.0), 1.0)
-    hi = np.minimum(np.maximum(pp.xi_hi / c, -1.0), 1.0)
-    g = (hi - lo) - (hi**3 - lo**3) / 3.0
-    q = lo * (1.0 - lo * lo) - hi * (1.0 - hi * hi)     # c dg/dc (0 where clipped)
-    gs = g.sum()
+    x = pp.xi_ends * (1.0 / (pp.ext1 * w ** (1.0 / 3.0)))
+    np.minimum(np.maximum(x, -1.0, out=x), 1.0, out=x)
+    x2 = x * x
+    u = x - x * x2 / 3.0                                # primitive of 1 - x^2
+    v = x - x * x2                                      # x (1 - x^2)
+    k = pp.idx.size
+    g = u[k:] - u[:k]
+    q = v[:k] - v[k:]                                   # c dg/dc (0 where clipped)
+    gs = _sum(g)
     f = g / gs
-    return f, (q - f * q.sum()) / (3.0 * gs)            # W df/dW = (c/3) df/dc
+    return f, (q - f * _sum(q)) / (3.0 * gs)            # W df/dW = (c/3) df/dc
 
 
 def _start(prob: PositionProblem, x: NDArray[np.float64] | None) -> tuple[dict, dict, NDArray, NDArray]:
@@ -170,7 +176,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
     W, M, e, c_h = prob.W, prob.M, prob.e, prob.c_h
     n = e.size
     branch, d, F, active = _start(prob, start)
-    diag = float(np.max(np.diagonal(M)))
+    diag = float(M.diagonal().max())
     tol_g = 1e-12 * diag * W
     n_cache: dict[tuple[int, ...], NDArray[np.float64]] = {}
     for it in range(1, MAX_STEPS + 1):
@@ -194,7 +200,7 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
                 N[k, k] -= c_h[k]
             n_cache[key] = N
         NF = N @ F
-        act_idx = np.flatnonzero(active)
+        act_idx = active.nonzero()[0]
         p = len(ell)
         m = p + act_idx.size
         Rw = np.empty((m, n))
@@ -206,19 +212,22 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
         Rw[p:] = N[act_idx]
         R[p:] = NF[act_idx] + e[act_idx]
         sj_of: dict[int, tuple[float, NDArray[np.float64]]] = {}
+        act_list = None
         for j, b in branch.items():
             if b != BEYOND:
                 continue
             r = prob.rows[j]
             Fj = F[r]
-            S = float(Fj.sum())
+            S = float(_sum(Fj))
             if S <= 0.0:
                 return None
             t = Fj @ N[r]                        # N symmetric: its own block's part is t[r]
             sig = NF[r] - t[r]
             sj = float(Fj @ sig) / S
             sj_of[j] = (sj, sig)
-            a, b = np.searchsorted(act_idx, (r.start, r.stop)) + p       # its rows (act_idx is sorted)
+            if act_list is None:
+                act_list = act_idx.tolist()
+            a, b = p + bisect_left(act_list, r.start), p + bisect_left(act_list, r.stop)   # its rows (sorted)
             t /= S
             t[r] = (sig - sj) / S
             own = Rw[a:b, r] + t[r]
@@ -237,12 +246,12 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
             J[m, k] = dw
         rhs = np.zeros((m + 1, 2))           # the Newton step and the tangent's dDelta/dW
         rhs[:m, 0] = -R
-        rhs[m] = W - F.sum(), 1.0
+        rhs[m] = W - _sum(F), 1.0
         lu, piv, both, info = dgesv(J, rhs, overwrite_a=1, overwrite_b=1)
         if info != 0:
             return None
         sol = both[:, 0]
-        step = float(np.max(np.abs(sol[p:m]), initial=0.0))
+        step = float(np.abs(sol[p:m]).max()) if m > p else 0.0
         for k, j in enumerate(ell):
             step = max(step, abs(1.5 * shapes[j][0] / d[j] * sol[k]))
         delta = float(sol[m])
@@ -281,7 +290,7 @@ def _last_step(prob: PositionProblem, ell: list[int], shapes: dict, d: dict, F: 
     p = len(ell)
     new = F[act_idx] + step[p:]
     dj = [d[j] + float(step[k]) for k, j in enumerate(ell)]
-    if np.any(new <= 0.0) or any(x <= 0.0 for x in dj):
+    if (new <= 0.0).any() or any(x <= 0.0 for x in dj):
         return
     F[act_idx] = new
     for k, j in enumerate(ell):
