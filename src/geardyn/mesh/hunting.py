@@ -266,34 +266,33 @@ def _batched(s: SliceSetup, gaps: NDArray[np.float64], W: float) -> tuple:
     it = np.zeros((M, n_pos), np.int64)
     fallback = 0
     sy = setup_systems(s)
-    hist: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []   # (loads (M, n_flat), approach (M,)) of the
-    for i in range(n_pos):                                              # last two positions
-        jj, kk, flat, C = sy.pair[i], sy.slice[i], sy.flat[i], sy.matrix[i]
-        E = gaps[:, i, jj, kk]
-        cand = _predicted_sets(hist, flat, C, E) if i else np.ones((M, flat.size), bool)
+    flat_loads = loads.reshape(M, n_pos, n_pairs * n_s)              # views: a point by its flat index
+    flat_gaps = gaps.reshape(M, n_pos, n_pairs * n_s)
+    for i in range(n_pos):
+        flat, C = sy.flat[i], sy.matrix[i]
+        E = flat_gaps[:, i, flat]
+        cand = (_predicted_sets(flat_loads[:, max(i - 2, 0):i], lte[:, max(i - 2, 0):i], flat, C, E) if i
+                else np.ones((M, flat.size), bool))
         sol = solve_batch(C, E, W, cand, inverse=sy.inverse(i))
-        loads[:, i, jj, kk] = sol.loads
+        flat_loads[:, i, flat] = sol.loads
         lte[:, i], nlte[:, i], k_t[:, i], it[:, i] = sol.approach, E.min(axis=1), sol.tangent, sol.rounds
         fallback += sol.fallback
-        F = np.zeros((M, n_pairs * n_s))
-        F[:, flat] = sol.loads
-        hist = [hist[-1], (F, sol.approach)] if hist else [(F, sol.approach)]
     return lte, nlte, k_t, loads, it, fallback
 
 
-def _predicted_sets(hist: list[tuple[NDArray[np.float64], NDArray[np.float64]]], flat: NDArray[np.intp],
+def _predicted_sets(loads: NDArray[np.float64], approach: NDArray[np.float64], flat: NDArray[np.intp],
                     C: NDArray[np.float64], E: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """The warm start of a position: the loads and the approach extrapolated linearly from the two previous
-    positions (from the last one alone after the first), ``F* = 2 F_-1 - F_-2``, ``delta* = 2 delta_-1 -
-    delta_-2``; a point is in the set where ``F* > 0`` or, for the others, where the gap that these loads give
-    at this position, ``C max(F*, 0) + e - delta*``, is negative (points new to the zone: no load, their gap
-    decides). Only the start of the exact solve: the result does not depend on it. On the paper's pair with
-    grade-6 errors this needs 1.43 block solves per mesh and position, against 1.93 when the signed slack
-    (load, or gap over its scale) is extrapolated instead, and 3.0 from the previous set plus the new points."""
-    F1, d1 = hist[-1][0][:, flat], hist[-1][1]
-    if len(hist) == 2:
-        F0, d0 = hist[0][0][:, flat], hist[0][1]
-        F1, d1 = 2.0 * F1 - F0, 2.0 * d1 - d0
+    """The warm start of a position from the loads (M, 1 or 2, n_flat) and approaches (M, 1 or 2) of the previous
+    ones: both extrapolated linearly (from the last one alone after the first), ``F* = 2 F_-1 - F_-2``,
+    ``delta* = 2 delta_-1 - delta_-2``; a point is in the set where ``F* > 0`` or, for the others, where the gap
+    that these loads give at this position, ``C max(F*, 0) + e - delta*``, is negative (points new to the zone:
+    no load, their gap decides). Only the start of the exact solve: the result does not depend on it. On the
+    paper's pair with grade-6 errors this needs 1.41 block solves per mesh and position, against 1.88 when the
+    signed slack (load, or gap over its scale) is extrapolated instead, and 3.0 from the previous set plus the
+    new points (``docs/errors_and_misalignment.md``)."""
+    F1, d1 = loads[:, -1, flat], approach[:, -1]
+    if loads.shape[1] == 2:
+        F1, d1 = 2.0 * F1 - loads[:, 0, flat], 2.0 * d1 - approach[:, 0]
     g = np.maximum(F1, 0.0) @ C + E - d1[:, None]
     return (F1 > 0.0) | (g < 0.0)
 
