@@ -30,7 +30,7 @@ LEVEL = {
 PEERS = {frozenset({"config", "output"})}
 # third-party packages that only one stage may import
 EDGE_LIBRARIES = {"pydantic": {"config"}, "matplotlib": {"output"}, "click": {"cli"},
-                  "dask": {"study"}, "distributed": {"study"}, "optuna": {"study"}}
+                  "dask": {"study"}, "distributed": {"study"}, "optuna": {"study"}, "numba": {"mesh"}}
 MAX_MODULE_LINES = 500
 MAX_FUNCTION_LINES = 80
 
@@ -186,7 +186,7 @@ def test_edge_libraries_stay_at_the_edges(library):
 
 def test_import_geardyn_is_light():
     code = ("import sys, geardyn; heavy = [m for m in ('pydantic', 'matplotlib', 'click', 'dask', 'distributed', "
-            "'optuna') if m in sys.modules]; "
+            "'optuna', 'numba') if m in sys.modules]; "
             "print(','.join(heavy))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "", f"import geardyn pulls in {out}"

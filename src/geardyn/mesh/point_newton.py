@@ -29,6 +29,7 @@ the converged branch; no central difference). ``None`` when no consistent state 
 
 from __future__ import annotations
 
+import os
 from bisect import bisect_left
 from dataclasses import dataclass
 from functools import cached_property
@@ -39,7 +40,8 @@ from scipy.linalg.lapack import dgesv
 
 from .point_pairs import PointPair
 
-__all__ = ["MAX_STEPS", "NEWTON_TOL", "NewtonPosition", "PositionProblem", "solve_point_position"]
+__all__ = ["MAX_STEPS", "NEWTON_TOL", "NewtonPosition", "PositionProblem", "solve_point_position",
+           "solve_point_position_numpy", "jit_available"]
 
 NEWTON_TOL = 1e-11
 """Convergence: largest load change of the last Newton step over W (the step is still applied:
@@ -162,9 +164,58 @@ def _start(prob: PositionProblem, x: NDArray[np.float64] | None) -> tuple[dict, 
     return branch, d, F, active
 
 
-# long function: one Newton loop (assembly, step, active-set updates) sharing its state
+def jit_available() -> bool:
+    """True when the compiled Newton (:mod:`geardyn.mesh.point_kernel`, the optional extra
+    ``geardyn[fast]``: Numba) is installed and not switched off by ``GEARDYN_NO_JIT=1``."""
+    if os.environ.get("GEARDYN_NO_JIT", "") not in ("", "0"):
+        return False
+    if not _KERNEL:
+        from .point_kernel import AVAILABLE, newton_kernel
+        _KERNEL.append(newton_kernel if AVAILABLE else None)     # Numba absent: the NumPy Newton
+    return _KERNEL[0] is not None
+
+
+_KERNEL: list = []                  # the compiled kernel once loaded (or None without Numba)
+
+
 def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | None = None) -> NewtonPosition | None:
-    """The position's loads, approach and tangent stiffness (module docstring), or None.
+    """The position's loads, approach and tangent stiffness (module docstring), or None: the
+    compiled kernel where available (:func:`jit_available`), else :func:`solve_point_position_numpy`
+    (the reference; both solve the same equations with the same steps)."""
+    if not jit_available():
+        return solve_point_position_numpy(prob, start)
+    n = prob.e.size
+    rows = prob.rows
+    P = len(rows)
+    bounds = np.empty((2, P), dtype=np.int64)
+    point = np.zeros(P, dtype=np.bool_)
+    cont = np.zeros(P, dtype=np.bool_)
+    par = np.zeros((5, P))                          # e0, kp, ext1, w_max, shift
+    xi = np.zeros((2, n))
+    for q, (j, r) in enumerate(rows.items()):
+        bounds[0, q], bounds[1, q] = r.start, r.stop
+        pp = prob.point.get(j)
+        if pp is not None:
+            point[q] = True
+            cont[q] = pp.cont is not None
+            par[:, q] = pp.e0, pp.kp, pp.ext1, pp.w_max, pp.shift
+            xi[0, r], xi[1, r] = pp.xi_lo, pp.xi_hi
+    x = np.empty(n) if start is None else np.ascontiguousarray(start, dtype=np.float64)
+    ok, delta, F, w, branch, tangent, it = _KERNEL[0](
+        np.ascontiguousarray(prob.M), prob.e, prob.c_h, float(prob.W), x, start is not None, bounds[0], bounds[1],
+        point, par[0], par[1], par[2], par[3], cont, par[4], xi[0], xi[1], NEWTON_TOL, EARLY_CHECK, MAX_STEPS)
+    if not ok:
+        return None
+    keys = list(rows)
+    return NewtonPosition(delta=float(delta), loads=F, w_pairs={j: float(w[q]) for q, j in enumerate(keys)},
+                          beyond={j: bool(branch[keys.index(j)] == BEYOND) for j in prob.point},
+                          tangent=float(tangent), iterations=int(it))
+
+
+# long function: one Newton loop (assembly, step, active-set updates) sharing its state
+def solve_point_position_numpy(prob: PositionProblem, start: NDArray[np.float64] | None = None) -> NewtonPosition | None:
+    """The position's loads, approach and tangent stiffness (module docstring), or None (the NumPy
+    reference of the compiled kernel).
 
     Parameters
     ----------
