@@ -113,3 +113,26 @@ def test_kept_laws_and_problems_give_the_cold_results(pair):
     ref = cold(shifted, 1000.0)
     assert np.array_equal(r.lte, ref.lte) and np.array_equal(r.loads, ref.loads)
     assert not np.allclose(r.lte, point_contact_cycle(pair, MODS, 1000.0, SMALL, setup=s, warn=False).lte, rtol=1e-6)
+
+
+def test_without_numba_the_numpy_newton_runs(pair, monkeypatch):
+    """Numba is optional (extra ``fast``): with it made unimportable, ``import geardyn`` and a point
+    cycle work, the compiled kernel is reported unavailable and the cycle gives exactly the numbers of
+    the NumPy Newton (GEARDYN_NO_JIT=1 in this process)."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import sys, warnings; sys.modules['numba'] = None; import numpy as np; "
+            "from conftest import paper_spec; from geardyn.gear import pair_geometry; "
+            "from geardyn.mesh import MeshModel, point_contact_cycle; from geardyn.mesh.point_newton import jit_available; "
+            "from test_point_newton import MODS, SMALL; warnings.simplefilter('ignore'); "
+            "r = point_contact_cycle(pair_geometry(paper_spec()), MODS, 1000.0, SMALL); "
+            "import json; print(json.dumps([jit_available(), r.lte.tolist()]))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=Path(__file__).parent).stdout
+    available, lte = json.loads(out)
+    monkeypatch.setenv("GEARDYN_NO_JIT", "1")
+    r = _cycle(pair, 1000.0)[0]
+    assert available is False and np.array_equal(np.array(lte), r.lte)
