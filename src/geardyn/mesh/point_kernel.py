@@ -195,40 +195,6 @@ def _jacobian(Rw, R, NF, F, W, d, wj, act_idx, ell, start, stop, f, wfp):  # pra
 
 
 @njit(cache=True)
-def _lu_solve(A, B):  # pragma: no cover - compiled
-    """Solve ``A X = B`` in place (``B`` becomes ``X``) by LU with partial pivoting; False on an
-    exactly zero pivot (as LAPACK's ``dgesv``)."""
-    n = A.shape[0]
-    for k in range(n):
-        piv = k
-        big = abs(A[k, k])
-        for i in range(k + 1, n):
-            if abs(A[i, k]) > big:
-                big, piv = abs(A[i, k]), i
-        if big == 0.0:
-            return False
-        if piv != k:
-            for c in range(n):
-                A[k, c], A[piv, c] = A[piv, c], A[k, c]
-            for c in range(B.shape[1]):
-                B[k, c], B[piv, c] = B[piv, c], B[k, c]
-        for i in range(k + 1, n):
-            l = A[i, k] / A[k, k]
-            if l != 0.0:
-                for c in range(k + 1, n):
-                    A[i, c] -= l * A[k, c]
-                for c in range(B.shape[1]):
-                    B[i, c] -= l * B[k, c]
-    for k in range(n - 1, -1, -1):
-        for c in range(B.shape[1]):
-            s = B[k, c]
-            for j in range(k + 1, n):
-                s -= A[k, j] * B[j, c]
-            B[k, c] = s / A[k, k]
-    return True
-
-
-@njit(cache=True)
 def _check(branch, d, F, active, NF, e, delta, sig, sj, wj, line_mask, start, stop, point, e0, kp,
            w_max, cont, shift, xi_lo, xi_hi, tol_g, margin):  # pragma: no cover - compiled
     """The complementarity and branch conditions at a converged state (as ``_check`` of the NumPy
@@ -338,7 +304,9 @@ def _loads(M, c_h, F, branch, d, wj, start, stop, kp, ext1, xi_lo, xi_hi, f, wfp
 @njit(cache=True)
 def newton_kernel(M, e, c_h, W, x, has_x, start, stop, point, e0, kp, ext1, w_max, cont, shift,
                   xi_lo, xi_hi, tol, early, max_steps):  # pragma: no cover - compiled
-    """One position (module docstring): ``(ok, delta, loads, w_pairs, branch, tangent, steps)``."""
+    """One position (module docstring): ``(ok, delta, loads, w_pairs, branch, tangent, steps)``; the
+    bordered system solved by LAPACK's LU (``np.linalg.solve``: ``dgesv``, as the NumPy Newton), a
+    singular one ends the solve without a result (as ``info != 0`` there)."""
     n, P = e.size, start.size
     branch, d, F, active = _start(W, x, has_x, start, stop, point, kp, w_max, cont)
     tol_g = 1e-12 * np.diag(M).max() * W
@@ -355,8 +323,10 @@ def newton_kernel(M, e, c_h, W, x, has_x, start, stop, point, e0, kp, ext1, w_ma
         Rw, R = _rows(N, NF, F, e, d, act_idx, ell, start, stop, e0, f)
         if not _beyond_rows(Rw, R, N, NF, F, act_idx, p, branch, start, stop, shift, sig, sj):
             break
-        J, sol = _jacobian(Rw, R, NF, F, W, d, wj, act_idx, ell, start, stop, f, wfp)
-        if not _lu_solve(J, sol):
+        J, rhs = _jacobian(Rw, R, NF, F, W, d, wj, act_idx, ell, start, stop, f, wfp)
+        try:
+            sol = np.linalg.solve(J, rhs)
+        except Exception:
             break
         step = 0.0
         for k in range(p, m):
