@@ -25,6 +25,11 @@ condition holds. The **tangent stiffness** is exact from the same matrix:
 ``dW/d delta = 1 / b`` with ``[[J, -1], [1^T G, 0]] [a; b] = [0; 1]`` (implicit function theorem on
 the converged branch; no central difference). ``None`` when no consistent state is found in
 :data:`MAX_STEPS` steps (the caller then uses the fixed point).
+
+:func:`solve_point_position` runs the compiled version of the same Newton
+(:mod:`geardyn.mesh.point_kernel`, the optional extra ``geardyn[fast]``: Numba) where it is installed
+and ``GEARDYN_NO_JIT`` is not set to ``1``, else :func:`solve_point_position_numpy`, the NumPy reference
+(both give the same steps and results to rounding, ``tests/test_point_kernel.py``).
 """
 
 from __future__ import annotations
