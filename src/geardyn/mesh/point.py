@@ -291,7 +291,7 @@ def _problem(i: int, point: dict[int, PointPair], st: PointSetting, laws: Positi
     hit = laws.memo.get("problem") if laws is not None else None
     if hit is not None:
         M, e, c_h, rows = hit
-        return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W)
+        return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W, memo=laws.memo)
     s = st.slices
     sy = setup_systems(s)
     jj, kk = sy.pair[i], sy.slice[i]
@@ -307,7 +307,8 @@ def _problem(i: int, point: dict[int, PointPair], st: PointSetting, laws: Positi
     e = s.gaps[i, jj, kk]
     if laws is not None:
         laws.memo["problem"] = (M, e, c_h, rows)
-    return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W)
+    return PositionProblem(M=M, e=e, c_h=c_h, rows=rows, point=point, W=st.W,
+                           memo=None if laws is None else laws.memo)
 
 
 def _record_newton(i: int, point: dict[int, PointPair], nw: NewtonPosition, state: _CycleState,

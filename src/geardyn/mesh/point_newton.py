@@ -78,6 +78,9 @@ class PositionProblem:
         The pairs with a point contact (with ``cont`` where ``w_max < W``).
     W : float
         Total load [N].
+    memo : dict, optional
+        Where the torque-independent arrays of the compiled kernel are kept (the position's laws'
+        memory, :mod:`geardyn.mesh.point_setup`: the same pairs, rows and point pairs each time).
     """
 
     M: NDArray[np.float64]
@@ -86,6 +89,7 @@ class PositionProblem:
     rows: dict[int, slice]
     point: dict[int, PointPair]
     W: float
+    memo: dict | None = None
 
     @cached_property
     def line_slices(self) -> NDArray[np.bool_]:
@@ -190,31 +194,48 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
     if not jit_available():
         return solve_point_position_numpy(prob, start)
     n = prob.e.size
-    rows = prob.rows
+    packed = prob.memo.get("kernel") if prob.memo is not None else None
+    if packed is None:
+        packed = _kernel_arrays(prob)
+        if prob.memo is not None:
+            prob.memo["kernel"] = packed
+    bounds, point, par, xi, keys, where = packed
+    cont = np.zeros(len(keys), dtype=np.bool_)
+    shift = np.zeros(len(keys))
+    for q, pp in where:                             # the load-dependent part: a line law beyond w_max
+        cont[q] = pp.cont is not None
+        shift[q] = pp.shift
+    x = np.empty(n) if start is None else np.ascontiguousarray(start, dtype=np.float64)
+    ok, delta, F, w, branch, tangent, it = _KERNEL[0](
+        np.ascontiguousarray(prob.M), prob.e, prob.c_h, float(prob.W), x, start is not None, bounds[0], bounds[1],
+        point, par[0], par[1], par[2], par[3], cont, shift, xi[0], xi[1], NEWTON_TOL, EARLY_CHECK, MAX_STEPS)
+    if not ok:
+        return None
+    return NewtonPosition(delta=float(delta), loads=F, w_pairs={j: float(w[q]) for q, j in enumerate(keys)},
+                          beyond={keys[q]: bool(branch[q] == BEYOND) for q, _ in where},
+                          tangent=float(tangent), iterations=int(it))
+
+
+def _kernel_arrays(prob: PositionProblem) -> tuple:
+    """The torque-independent kernel arrays of a position: pair ranges, point flags, the shape-law
+    parameters (e0, kp, ext1, w_max), the slice ends along the line, the pair keys, and
+    ``(q, PointPair)`` of the point pairs."""
+    n, rows = prob.e.size, prob.rows
     P = len(rows)
     bounds = np.empty((2, P), dtype=np.int64)
     point = np.zeros(P, dtype=np.bool_)
-    cont = np.zeros(P, dtype=np.bool_)
-    par = np.zeros((5, P))                          # e0, kp, ext1, w_max, shift
+    par = np.zeros((4, P))
     xi = np.zeros((2, n))
+    where = []
     for q, (j, r) in enumerate(rows.items()):
         bounds[0, q], bounds[1, q] = r.start, r.stop
         pp = prob.point.get(j)
         if pp is not None:
             point[q] = True
-            cont[q] = pp.cont is not None
-            par[:, q] = pp.e0, pp.kp, pp.ext1, pp.w_max, pp.shift
+            par[:, q] = pp.e0, pp.kp, pp.ext1, pp.w_max
             xi[0, r], xi[1, r] = pp.xi_lo, pp.xi_hi
-    x = np.empty(n) if start is None else np.ascontiguousarray(start, dtype=np.float64)
-    ok, delta, F, w, branch, tangent, it = _KERNEL[0](
-        np.ascontiguousarray(prob.M), prob.e, prob.c_h, float(prob.W), x, start is not None, bounds[0], bounds[1],
-        point, par[0], par[1], par[2], par[3], cont, par[4], xi[0], xi[1], NEWTON_TOL, EARLY_CHECK, MAX_STEPS)
-    if not ok:
-        return None
-    keys = list(rows)
-    return NewtonPosition(delta=float(delta), loads=F, w_pairs={j: float(w[q]) for q, j in enumerate(keys)},
-                          beyond={j: bool(branch[keys.index(j)] == BEYOND) for j in prob.point},
-                          tangent=float(tangent), iterations=int(it))
+            where.append((q, pp))
+    return bounds, point, par, xi, list(rows), where
 
 
 # long function: one Newton loop (assembly, step, active-set updates) sharing its state
