@@ -34,7 +34,7 @@ ZERO, ELLIPSE, BEYOND, LINE = 0, 1, 2, -1
 
 
 @njit(cache=True)
-def _shape(xi_lo, xi_hi, a, b, ext1, w, f, wfp):  # pragma: no cover - compiled
+def _shape(xi_lo, xi_hi, a, b, ext1, w, f, wfp):
     """Load shape ``f`` and ``W df/dW`` of one ellipse pair at ``w > 0`` into ``f[a:b]``, ``wfp[a:b]``."""
     s = 1.0 / (ext1 * w ** (1.0 / 3.0))
     gs = 0.0
@@ -54,7 +54,7 @@ def _shape(xi_lo, xi_hi, a, b, ext1, w, f, wfp):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _start(W, x, has_x, start, stop, point, kp, w_max, cont):  # pragma: no cover - compiled
+def _start(W, x, has_x, start, stop, point, kp, w_max, cont):
     """Branches, ellipse approaches, loads and contact set from the start loads ``x`` (as ``_start``
     of the NumPy Newton)."""
     n = x.size
@@ -94,7 +94,7 @@ def _start(W, x, has_x, start, stop, point, kp, w_max, cont):  # pragma: no cove
 
 
 @njit(cache=True)
-def _rows(N, NF, F, e, d, act_idx, ell, start, stop, e0, f):  # pragma: no cover - compiled
+def _rows(N, NF, F, e, d, act_idx, ell, start, stop, e0, f):
     """Residual rows ``R`` and their derivatives in the loads ``Rw`` (m, n): one row per ellipse
     pair, one per contact slice (the line law, before the correction of the beyond pairs)."""
     n = e.size
@@ -119,7 +119,7 @@ def _rows(N, NF, F, e, d, act_idx, ell, start, stop, e0, f):  # pragma: no cover
 
 
 @njit(cache=True)
-def _beyond_rows(Rw, R, N, NF, F, act_idx, p, branch, start, stop, shift, sig, sj):  # pragma: no cover
+def _beyond_rows(Rw, R, N, NF, F, act_idx, p, branch, start, stop, shift, sig, sj):
     """The rows of the contact slices of the pairs beyond their fit limit: the continued line law
     with the coupling contracted with the pair's load shares; ``sig``, ``sj`` kept for the check.
     False if such a pair carries nothing."""
@@ -161,7 +161,7 @@ def _beyond_rows(Rw, R, N, NF, F, act_idx, p, branch, start, stop, shift, sig, s
 
 
 @njit(cache=True)
-def _jacobian(Rw, R, NF, F, W, d, wj, act_idx, ell, start, stop, f, wfp):  # pragma: no cover
+def _jacobian(Rw, R, NF, F, W, d, wj, act_idx, ell, start, stop, f, wfp):
     """The bordered system ``[[J, -1], [1^T G, 0]]`` and its two right-hand sides (the Newton
     step, the tangent's ``dDelta/dW``)."""
     p = ell.size
@@ -196,7 +196,7 @@ def _jacobian(Rw, R, NF, F, W, d, wj, act_idx, ell, start, stop, f, wfp):  # pra
 
 @njit(cache=True)
 def _check(branch, d, F, active, NF, e, delta, sig, sj, wj, line_mask, start, stop, point, e0, kp,
-           w_max, cont, shift, xi_lo, xi_hi, tol_g, margin):  # pragma: no cover - compiled
+           w_max, cont, shift, xi_lo, xi_hi, tol_g, margin):
     """The complementarity and branch conditions at a converged state (as ``_check`` of the NumPy
     Newton); updates the state, True if anything changed."""
     gap = NF + e - delta
@@ -241,7 +241,7 @@ def _check(branch, d, F, active, NF, e, delta, sig, sj, wj, line_mask, start, st
 
 
 @njit(cache=True)
-def _apply(sol, p, m, ell, act_idx, branch, d, F, active, start, stop):  # pragma: no cover - compiled
+def _apply(sol, p, m, ell, act_idx, branch, d, F, active, start, stop):
     """Apply a Newton step; drop the slices (and pairs) it leaves without load."""
     for k in range(p):
         q = ell[k]
@@ -260,7 +260,7 @@ def _apply(sol, p, m, ell, act_idx, branch, d, F, active, start, stop):  # pragm
 
 
 @njit(cache=True)
-def _last_step(sol, p, ell, act_idx, d, F, wj, start, stop, kp, ext1, xi_lo, xi_hi, f, wfp):  # pragma: no cover
+def _last_step(sol, p, ell, act_idx, d, F, wj, start, stop, kp, ext1, xi_lo, xi_hi, f, wfp):
     """Apply the converged (tiny) Newton step unless it would empty a contact."""
     for k in range(act_idx.size):
         if F[act_idx[k]] + sol[p + k, 0] <= 0.0:
@@ -280,7 +280,7 @@ def _last_step(sol, p, ell, act_idx, d, F, wj, start, stop, kp, ext1, xi_lo, xi_
 
 
 @njit(cache=True)
-def _loads(M, c_h, F, branch, d, wj, start, stop, kp, ext1, xi_lo, xi_hi, f, wfp):  # pragma: no cover
+def _loads(M, c_h, F, branch, d, wj, start, stop, kp, ext1, xi_lo, xi_hi, f, wfp):
     """The loads of the current branches, ``N`` (``M`` without the ellipse pairs' Hertz line term)
     and ``N F``; returns the ellipse pairs."""
     P = start.size
@@ -303,10 +303,34 @@ def _loads(M, c_h, F, branch, d, wj, start, stop, kp, ext1, xi_lo, xi_hi, f, wfp
 
 @njit(cache=True)
 def newton_kernel(M, e, c_h, W, x, has_x, start, stop, point, e0, kp, ext1, w_max, cont, shift,
-                  xi_lo, xi_hi, tol, early, max_steps):  # pragma: no cover - compiled
-    """One position (module docstring): ``(ok, delta, loads, w_pairs, branch, tangent, steps)``; the
-    bordered system solved by LAPACK's LU (``np.linalg.solve``: ``dgesv``, as the NumPy Newton), a
-    singular one ends the solve without a result (as ``info != 0`` there)."""
+                  xi_lo, xi_hi, tol, early, max_steps):
+    """One position (module docstring): ``(ok, delta, loads, w_pairs, branch, tangent, steps)``.
+
+    Parameters
+    ----------
+    M : ndarray (n, n)
+        Compliance of the position's slices [m/N] (:class:`geardyn.mesh.point_newton.PositionProblem`).
+    e, c_h : ndarray (n,)
+        Initial gaps [m], Hertz line compliances [m/N].
+    W : float
+        Total load [N].
+    x : ndarray (n,), has_x : bool
+        Start loads [N] (used when ``has_x``; else ``W`` shared equally by the pairs).
+    start, stop, point, e0, kp, ext1, w_max, cont, shift, xi_lo, xi_hi
+        The pairs and their shape laws (module docstring; SI: m, N/m^1.5, m at 1 N, N, m).
+    tol, early, max_steps
+        ``NEWTON_TOL``, ``EARLY_CHECK`` (over ``W``), ``MAX_STEPS`` of the NumPy Newton.
+
+    Returns
+    -------
+    ok : bool (False: no consistent state), delta [m], loads (n,) [N], w_pairs (P,) [N], branch (P,),
+    tangent ``dW/d delta`` [N/m], steps.
+
+    Notes
+    -----
+    The bordered system is solved by LAPACK's LU (``np.linalg.solve``: ``dgesv``, as in the NumPy
+    Newton); a singular one (or one with non-finite entries) ends the solve without a result (as
+    ``info != 0`` there; the caller then uses the fixed point)."""
     n, P = e.size, start.size
     branch, d, F, active = _start(W, x, has_x, start, stop, point, kp, w_max, cont)
     tol_g = 1e-12 * np.diag(M).max() * W
