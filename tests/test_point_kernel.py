@@ -54,7 +54,6 @@ def _compare(monkeypatch, run):
             run()
     assert seen["n"] > 0
     assert seen["lte"] <= 1e-12 and seen["tan"] <= 1e-12 and seen["load"] <= 1e-12, seen
-    print({k: v for k, v in seen.items()})
     return seen
 
 
