@@ -206,6 +206,8 @@ def solve_point_position(prob: PositionProblem, start: NDArray[np.float64] | Non
         cont[q] = pp.cont is not None
         shift[q] = pp.shift
     x = np.empty(n) if start is None else np.ascontiguousarray(start, dtype=np.float64)
+    if x.shape != (n,):                             # the kernel does not check its indices
+        raise ValueError(f"start loads of shape {x.shape}, the position has {n} points")
     ok, delta, F, w, branch, tangent, it = _KERNEL[0](
         np.ascontiguousarray(prob.M), prob.e, prob.c_h, float(prob.W), x, start is not None, bounds[0], bounds[1],
         point, par[0], par[1], par[2], par[3], cont, shift, xi[0], xi[1], NEWTON_TOL, EARLY_CHECK, MAX_STEPS)
