@@ -11,7 +11,8 @@ the finite-element bodies and their computed coupling):
 * a 20-torque Harris map,
 * the straightforward reference implementation of tests/mesh_reference.py (per-point compliance
   calls, plain active set) on the first 8 positions of the same grid, scaled to 64 positions,
-* the point-contact cycle, and the line cycle with the Weber-Banaschek Hertz law,
+* the point-contact cycle (with the compiled Newton kernel when Numba is installed, and then also with the
+  NumPy Newton), and the line cycle with the Weber-Banaschek Hertz law,
 * the hunting-tooth cycle (147 meshes) with ISO 1328-1 grade-6 errors on both gears against one mesh
   cycle (target: under 20 x; :func:`hunting_cost`),
 
@@ -138,8 +139,21 @@ def main() -> None:
     tp = interleaved({"point": lambda: mesh_cycle(pair, mods, torque, point),
                       "line": lambda: mesh_cycle(pair, mods, torque, model),
                       "wb": lambda: mesh_cycle(pair, mods, torque, wb)}, n=5)
+    from geardyn.mesh.point_newton import jit_available
+
+    path = "compiled Newton kernel (geardyn[fast])" if jit_available() else "NumPy Newton (no Numba)"
     print(f"point-contact mesh cycle   : {tp['point'] * 1e3:8.1f} ms ({tp['point'] / tp['line']:.2f} x the line cycle "
-          f"{tp['line'] * 1e3:.1f} ms, interleaved; target <= 1.3 x)")
+          f"{tp['line'] * 1e3:.1f} ms, interleaved; target <= 1.3 x; {path})")
+    if jit_available():
+        def numpy_point():
+            os.environ["GEARDYN_NO_JIT"] = "1"
+            try:
+                mesh_cycle(pair, mods, torque, point)
+            finally:
+                del os.environ["GEARDYN_NO_JIT"]
+        tn = interleaved({"numpy": numpy_point, "line": lambda: mesh_cycle(pair, mods, torque, model)}, n=5)
+        print(f"  with the NumPy Newton    : {tn['numpy'] * 1e3:8.1f} ms ({tn['numpy'] / tn['line']:.2f} x the line cycle, "
+              "GEARDYN_NO_JIT=1)")
     print(f"Weber-Banaschek line cycle : {tp['wb'] * 1e3:8.1f} ms ({tp['wb'] / tp['line']:.2f} x the linear Hertz cycle)")
     print(f"auto (the example's choice): {mesh_cycle(pair, mods, torque, case.mesh_model).contact_reason}")
     hunting_cost(case)
