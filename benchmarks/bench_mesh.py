@@ -161,7 +161,7 @@ def main() -> None:
 
 def hunting_cost(case) -> None:
     """The hunting-tooth cycle of the paper's pair (lcm(21, 49) = 147 meshes) with grade-6 errors and a runout
-    against one mesh cycle, both with their own slice setup (warm FE cache), best of 3, interleaved; and the
+    against one mesh cycle, both with their own slice setup (warm FE cache), best of 5, interleaved; and the
     same without the setup (the batched solve over the meshes alone against the cycle's)."""
     pair, mods, torque = case.pair, case.modifications, case.operating.torque
     model = replace(case.mesh_model, contact="line")
@@ -172,7 +172,7 @@ def hunting_cost(case) -> None:
     t = interleaved({"mesh": lambda: mesh_cycle(pair, mods, torque, model),
                      "hunting": lambda: hunting_cycle(pair, mods, devs, torque, model),
                      "mesh_solve": lambda: mesh_cycle(pair, mods, torque, model, setup=setup),
-                     "hunting_solve": lambda: hunting_cycle(pair, mods, devs, torque, model, setup=setup)}, n=3)
+                     "hunting_solve": lambda: hunting_cycle(pair, mods, devs, torque, model, setup=setup)}, n=5)
     h = hunting_cycle(pair, mods, devs, torque, model, setup=setup)
     print(f"hunting cycle, 147 meshes  : {t['hunting']:8.2f} s ({t['hunting'] / t['mesh']:.1f} x one mesh cycle "
           f"{t['mesh'] * 1e3:.1f} ms; target < 20 x); with the setup given: {t['hunting_solve']:.2f} s "
