@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics import CampbellResult
-from .common import subplots
+from .common import save_png, subplots
 
 __all__ = ["plot_campbell"]
 
@@ -54,6 +54,4 @@ def plot_campbell(result: CampbellResult, path: str | Path, title: str = "Campbe
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path)
-    return path
+    return save_png(fig, path, dpi=fig.dpi)

@@ -10,7 +10,7 @@ import csv
 from pathlib import Path
 from typing import Any
 
-__all__ = ["format_table", "subplots", "write_rows_csv"]
+__all__ = ["format_table", "save_png", "subplots", "write_rows_csv"]
 
 
 def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None = None,
@@ -20,6 +20,13 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | N
 
     fig = Figure(figsize=figsize, dpi=dpi)
     return fig, fig.subplots(nrows, ncols, sharex=sharex)
+
+
+def save_png(fig: Any, path: Path, dpi: float = 120) -> Path:
+    """Lay out ``fig`` tightly and write it to ``path`` as PNG at ``dpi``; returns ``path``."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    return path
 
 
 def write_rows_csv(path: Path, rows: list[dict[str, Any]]) -> Path:

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..drivetrain import AXES
 from ..dynamics import ModalResult
-from .common import format_table, subplots, write_rows_csv
+from .common import format_table, save_png, subplots, write_rows_csv
 
 __all__ = ["write_dynamics_outputs", "write_sweep_outputs", "modes_document", "modes_table", "dynamics_table",
            "write_time_series_csv", "write_force_csvs", "campbell_speeds", "write_forced_response_outputs",
@@ -140,9 +140,7 @@ def _plot_traces(path: Path, result) -> Path:
     axs[-1].grid(alpha=0.3)
     fig.suptitle(f"steady response at {result.speed_rpm:.6g} rpm (mesh {result.mesh_frequency:.6g} Hz), "
                  f"dynamic factor {result.dynamic_factor:.3f}", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    return save_png(fig, path, dpi=110)
 
 
 def _plot_spectra(path: Path, result) -> Path:
@@ -170,9 +168,7 @@ def _plot_spectra(path: Path, result) -> Path:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=3, loc="upper right")
     axs[-1].set_xlabel("frequency [Hz]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    return save_png(fig, path, dpi=110)
 
 
 def write_dynamics_outputs(result, out_dir: Path, campbell=None) -> list[Path]:
@@ -283,9 +279,7 @@ def _plot_bode(path: Path, result, max_plotted: int) -> Path:
             ax.grid(alpha=0.3)
         ax_a.legend(fontsize=6, ncol=4, loc="upper left")
     axs[-1].set_xlabel("speed [rpm]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    return save_png(fig, path, dpi=110)
 
 
 def static_table(result) -> str:

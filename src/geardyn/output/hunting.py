@@ -14,7 +14,7 @@ import numpy as np
 
 from ..drivetrain import HuntingResponse
 from ..mesh import HuntingResult
-from .common import subplots, write_rows_csv
+from .common import save_png, subplots, write_rows_csv
 
 __all__ = ["hunting_rows", "load_factor_rows", "order_rows", "plot_histograms", "write_hunting_outputs",
            "write_hunting_response"]
@@ -87,9 +87,7 @@ def _plot_hunting(path: Path, h: HuntingResult) -> Path:
     ax2.set_xlabel("pinion revolutions")
     ax2.grid(True, alpha=0.3)
     ax1.set_title(f"Hunting-tooth cycle: {h.n_meshes} meshes, T1 = {h.torque:g} N m")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    return path
+    return save_png(fig, path)
 
 
 def _plot_orders(path: Path, h: HuntingResult) -> Path:
@@ -103,9 +101,7 @@ def _plot_orders(path: Path, h: HuntingResult) -> Path:
     ax.set_title(f"Loaded TE spectrum over the hunting period (resolution {z1 / h.n_meshes:.4g} orders; mesh order "
                  f"{z1})")
     ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    return path
+    return save_png(fig, path)
 
 
 def write_hunting_outputs(h: HuntingResult, out_dir: Path) -> list[Path]:
@@ -131,9 +127,7 @@ def plot_histograms(path: Path, values: Mapping[str, Sequence[float]], xlabel: s
     ax.grid(True, alpha=0.3)
     if len(data) > 1:
         ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    return path
+    return save_png(fig, path)
 
 
 def write_hunting_response(r: HuntingResponse, out_dir: Path, channels: Sequence[str] | None = None) -> list[Path]:

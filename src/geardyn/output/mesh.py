@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from ..mesh import ARCSEC_PER_RAD, HarrisMap, MeshResult
-from .common import format_table, subplots, write_rows_csv
+from .common import format_table, save_png, subplots, write_rows_csv
 
 __all__ = ["ARCSEC_PER_RAD", "mesh_rows", "mesh_table", "plot_xy", "write_harris_outputs", "write_mesh_outputs"]
 
@@ -79,9 +79,7 @@ def plot_xy(path: Path, x, ys: dict[str, Any], xlabel: str, ylabel: str, title: 
     ax.grid(True, alpha=0.3)
     if len(ys) > 1:
         ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    return path
+    return save_png(fig, path)
 
 
 def _load_map(path: Path, res: MeshResult) -> Path:
@@ -97,9 +95,7 @@ def _load_map(path: Path, res: MeshResult) -> Path:
     ax.set_xlabel("face position z [mm]")
     ax.set_ylabel("pinion roll distance [mm]")
     ax.set_title(f"Load intensity over the pinion flank, T1 = {res.torque:g} N m")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    return path
+    return save_png(fig, path)
 
 
 def write_mesh_outputs(res: MeshResult, out_dir: Path, extra: dict[str, Any] | None = None) -> list[Path]:

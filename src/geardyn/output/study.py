@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from .common import subplots
+from .common import save_png, subplots
 
 __all__ = ["plot_pareto"]
 
@@ -26,6 +26,4 @@ def plot_pareto(path: Path, points: Any, front: Any, xlabel: str, ylabel: str) -
     ax.set_title("Pareto front (both objectives minimised)")
     ax.grid(True, alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    return path
+    return save_png(fig, path)
